@@ -21,7 +21,7 @@ their constitutive laws. Conventions (power flows along the bond's half arrow):
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import sympy
 
@@ -56,7 +56,7 @@ ATTRIBUTES: dict[str, tuple[str, ...]] = {
 junctions)."""
 
 
-@dataclass
+@dataclass(slots=True)
 class Element:
     """One element of a bond graph.
 
@@ -79,7 +79,6 @@ class Element:
     law: str | None = None
     value: sympy.Expr | sympy.Matrix | None = None
     input: str | None = None
-    meta: dict = field(default_factory=dict)
 
     @property
     def is_junction(self) -> bool:
@@ -115,7 +114,7 @@ class Element:
         return f"{self.kind} {self.name}: {self.law} = {self.value}"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Bond:
     """A power bond from ``tail`` to ``head`` (the half arrow points at ``head``).
 

@@ -1,7 +1,9 @@
 """The bond graph: elements, power bonds, parameters, inputs, signals, outputs and sub-models.
 
-The graph is stored on a :class:`networkx.MultiDiGraph` (nodes are element names, edges are
-bonds keyed by bond id, pointing in the direction of positive power). Sub-models are bond graphs
+Elements and bonds are kept in plain dicts and lists with an incidence list per element (the
+causality and equation walks need nothing else); :attr:`BondGraph.nx` gives the same graph as a
+:class:`networkx.MultiDiGraph` (nodes are element names, edges are bonds keyed by bond id,
+pointing in the direction of positive power), built on first use after a change. Sub-models are bond graphs
 with named ports; :meth:`BondGraph.add_submodel` flattens an instance into the parent with
 hierarchical dot-separated names (``"bogie1.frame.mass"``).
 
@@ -105,11 +107,10 @@ class BondGraph:
         self._incident: dict[str, list[int]] = {}
         self._bond_lists: dict[str, tuple[Bond, ...]] = {}  # cache of bonds_of, cleared by connect
         self._parsed: dict[str, sympy.Expr] = {}  # expression text → parsed (names never change meaning)
-        self._nx = nx.MultiDiGraph(name=self.name)
+        self._nx: nx.MultiDiGraph | None = None  # built on demand by the ``nx`` property
         self._aliases: dict[str, str] = {}
         self._symbols: dict[str, sympy.Symbol] = {}
-        for element in self.elements.values():
-            self._nx.add_node(element.name, element=element)
+        self._dynamic_check: dict[sympy.Expr, str | None] = {}  # expression → first signal/input it uses
 
     # ------------------------------------------------------------------ structure
     @property
@@ -119,8 +120,17 @@ class BondGraph:
 
     @property
     def nx(self) -> nx.MultiDiGraph:
-        """The underlying networkx graph (nodes: element names; edges keyed by bond id)."""
-        return self._nx
+        """The graph as a networkx ``MultiDiGraph`` (nodes: element names with attribute
+        ``element``; edges tail → head keyed by bond id with attribute ``bond``).
+
+        Built on first use after a change; treat it as a read-only view.
+        """
+        graph = self._nx
+        if graph is None or graph.number_of_nodes() != len(self.elements) or graph.number_of_edges() != len(self._bonds):
+            graph = self._nx = nx.MultiDiGraph(name=self.name)
+            graph.add_nodes_from((name, {"element": element}) for name, element in self.elements.items())
+            graph.add_edges_from((b.tail, b.head, b.id, {"bond": b}) for b in self._bonds)
+        return graph
 
     def bonds_of(self, element: str) -> tuple[Bond, ...]:
         """Bonds attached to ``element``, in order of creation."""
@@ -255,8 +265,9 @@ class BondGraph:
             raise ModelError(f"element {name!r}: unknown kind {kind!r}; use one of {' '.join(KINDS)}")
         self._claim(name, "element")
         allowed = ATTRIBUTES[kind]
-        unknown = sorted(set(attributes) - set(allowed))
+        unknown = [a for a in attributes if a not in allowed]
         if unknown:
+            unknown.sort()
             raise ModelError(
                 f"element {name!r} ({kind}): unknown attribute {unknown[0]!r}; allowed: {', '.join(allowed) or 'none'}"
             )
@@ -279,13 +290,12 @@ class BondGraph:
             else:
                 element.value = self.expression(raw, f"element {name!r}", signals=kind in ("MSe", "MSf", "MTF", "MGY"))
         self.elements[name] = element
-        self._nx.add_node(name, element=element)
         return element
 
     def expression(self, raw: Any, where: str, signals: bool = True) -> sympy.Expr:
         """Parse ``raw`` (number, name, expression string or sympy expression) against this graph."""
         if isinstance(raw, sympy.Basic):
-            unknown = sorted(str(s) for s in raw.free_symbols if str(s) not in self._symbols)
+            unknown = sorted(s.name for s in raw.free_symbols if s.name not in self._symbols)
             if unknown:
                 raise ExpressionError(f"{where}: unknown name {unknown[0]!r}; declare it as a parameter first")
             expr = raw
@@ -297,10 +307,16 @@ class BondGraph:
         else:
             expr = parse_expression(raw, self._resolver(where), where)
         if not signals:
-            used = sorted(str(s) for s in expr.free_symbols if str(s) in self.signals or str(s) in self.inputs)
-            if used:
+            if expr in self._dynamic_check:
+                used = self._dynamic_check[expr]
+            else:
+                names = sorted(s.name for s in expr.free_symbols if s.name in self.signals or s.name in self.inputs)
+                used = names[0] if names else None
+                if isinstance(raw, str):  # names never change meaning once declared, so text results can be kept
+                    self._dynamic_check[expr] = used
+            if used is not None:
                 raise ExpressionError(
-                    f"{where}: {used[0]!r} is a signal/input; only modulated elements (MSe, MSf, MTF, MGY) may use signals"
+                    f"{where}: {used!r} is a signal/input; only modulated elements (MSe, MSf, MTF, MGY) may use signals"
                 )
         return expr
 
@@ -353,7 +369,6 @@ class BondGraph:
         self._incident.setdefault(h, []).append(bond.id)
         self._bond_lists.pop(t, None)
         self._bond_lists.pop(h, None)
-        self._nx.add_edge(t, h, key=bond.id, bond=bond)
         return bond
 
     def find_bond(self, reference: Any, where: str = "reference") -> Bond:
@@ -365,9 +380,10 @@ class BondGraph:
         if isinstance(reference, (list, tuple)) and len(reference) == 2:
             a = self.resolve_node(reference[0], where)
             b = self.resolve_node(reference[1], where)
-            found = [self._nx.edges[a, b, k]["bond"] for k in self._nx[a][b]] if self._nx.has_edge(a, b) else []
-            if not found and self._nx.has_edge(b, a):
-                found = [self._nx.edges[b, a, k]["bond"] for k in self._nx[b][a]]
+            attached = self.bonds_of(a)
+            found = [bond for bond in attached if bond.tail == a and bond.head == b]
+            if not found:
+                found = [bond for bond in attached if bond.tail == b and bond.head == a]
             if len(found) == 1:
                 return found[0]
             if not found:
@@ -423,14 +439,13 @@ class BondGraph:
             self._claim(new.name, "signal")
             mapping[sympy.Symbol(signal.name, real=True)] = sympy.Symbol(new.name, real=True)
         for ename, element in submodel.elements.items():
-            new = Element(prefix + ename, element.kind, element.law, None, None, dict(element.meta))
+            new = Element(prefix + ename, element.kind, element.law)
             self._claim(new.name, "element")
             if element.value is not None:
                 new.value = element.value.xreplace(mapping)
             if element.input is not None:
                 new.input = input_map[element.input]
             self.elements[new.name] = new
-            self._nx.add_node(new.name, element=new)
         for alias, node in submodel._aliases.items():
             self._aliases[prefix + alias] = prefix + node
         for pname, node in submodel.ports.items():

@@ -1,6 +1,6 @@
 """Reference models and helpers shared by the code-generation tests.
 
-The graphs follow the core tests' reference models (``tests/reference_graphs.py``), plus a hanging mass
+The graphs follow the core tests' reference models (``tests/support/reference_graphs.py``), plus a hanging mass
 (a constant weight source) and a pendulum large enough to keep an implicit mass matrix.
 """
 

@@ -36,7 +36,7 @@ print(json.dumps(out, sort_keys=True))
 
 
 def _digests(seed: str) -> dict:
-    env = dict(os.environ, PYTHONHASHSEED=seed, PYTHONPATH=os.pathsep.join([str(HERE), str(HERE.parent), str(ROOT)]))
+    env = dict(os.environ, PYTHONHASHSEED=seed, PYTHONPATH=os.pathsep.join([str(HERE), str(HERE.parent / "support"), str(ROOT)]))
     result = subprocess.run([sys.executable, "-c", DIGEST], capture_output=True, text=True, env=env, timeout=600)
     assert result.returncode == 0, result.stderr
     return json.loads(result.stdout)
