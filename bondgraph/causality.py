@@ -21,6 +21,7 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass, field
 
+from .collection import paused_collection
 from .elements import FIELDS, Bond
 from .errors import CausalityError
 from .graph import BondGraph
@@ -83,6 +84,7 @@ class CausalityAssignment:
         return self.report()
 
 
+@paused_collection
 def assign_causality(graph: BondGraph) -> CausalityAssignment:
     """Assign causality to every bond of ``graph`` by SCAP.
 

@@ -28,7 +28,6 @@ each 1-junction whose displacement is used as a signal or output.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -36,6 +35,7 @@ import numpy as np
 import sympy
 
 from .causality import CausalityAssignment, assign_causality
+from .collection import paused_collection
 from .elements import Bond
 from .errors import EquationError, ModelError
 from .graph import BondGraph, Signal
@@ -102,6 +102,7 @@ class Formulation:
         False when a modulus or a modulated source is not linear in the signals.
     """
 
+    @paused_collection
     def __init__(self, graph: BondGraph, causality: CausalityAssignment | None = None) -> None:
         self.graph = graph
         self.causality = causality if causality is not None else assign_causality(graph)
@@ -120,9 +121,18 @@ class Formulation:
         self._signal_terms = {name: self._signal_term(sig) for name, sig in self._signals.items()}
         self._signal_symbol = {graph._symbols[name]: name for name in graph.signals}
         self._make_equations()
+        # only a modulated TF/GY carries signals in its coefficients (model checks keep them out of
+        # every other constitutive value): without one, dependencies are the referenced variables
+        dynamic = set(self._signal_symbol) | set(self._input_symbol)
+        self._modulated_coefficients = any(
+            e.kind in ("MTF", "MGY") and e.value.free_symbols & dynamic for e in graph.elements.values()
+        )
         self.linear = self._is_linear()
-        self._deps = {var: self._dependencies(var) for var in self._equations}
-        self._order = _evaluation_order(self._equations, self._deps.__getitem__)
+        if self._modulated_coefficients:
+            self._deps = {var: self._dependencies(var) for var in self._equations}
+        else:
+            self._deps = {var: [t.ref for t in terms if t.kind == "var" or t.kind == "dvar"] for var, terms in self._equations.items()}
+        self._order = _evaluation_order(self._equations, self._deps)
         self._table: _CoefficientTable | None = None
 
     # ------------------------------------------------------------------ states and signals
@@ -391,7 +401,7 @@ class Formulation:
     def _is_linear(self) -> bool:
         for terms in self._equations.values():
             for t in terms:
-                if t.kind == "nonlinear" or self._signals_in(t.coefficient):
+                if t.kind == "nonlinear" or self._modulated_coefficients and self._signals_in(t.coefficient):
                     return False
         return True
 
@@ -410,29 +420,16 @@ class Formulation:
     def _walk(self, algebra: _Algebra) -> tuple[dict[Var, Any], list[Any]]:
         values: dict[Var, Any] = {}
 
-        def term_value(t: _Term):
-            if t.kind == "var":
-                return values[t.ref]
-            if t.kind == "basis":
-                return algebra.basis(t.ref)
-            if t.kind == "dvar":
-                return algebra.derivative(values[t.ref], t.ref, self)
-            raise AssertionError(t.kind)
-
         def evaluate(terms: list[_Term]):
-            total = algebra.zero()
-            for t in terms:
-                if t.kind == "nonlinear":
-                    total = algebra.add(total, algebra.expression(t.coefficient, values, self))
-                else:
-                    total = algebra.add(total, algebra.scale(term_value(t), algebra.coefficient(t.coefficient, values, self)))
-            return total
+            return algebra.combine(terms, values, self)
 
+        deps = self._deps
+        equations = self._equations
         for block in self._order:
-            if len(block) == 1 and block[0] not in self._deps[block[0]]:
-                values[block[0]] = evaluate(self._equations[block[0]])
+            if len(block) == 1 and block[0] not in deps[block[0]]:
+                values[block[0]] = algebra.combine(equations[block[0]], values, self)
             else:
-                values.update(algebra.solve_loop(block, self._equations, values, evaluate, self))
+                values.update(algebra.solve_loop(block, equations, values, evaluate, self))
         rates = [evaluate(terms) for terms in self._rates]
         return values, rates
 
@@ -508,6 +505,7 @@ class Formulation:
                         data.append(matrix[a, b])
         return sparse.csr_array((data, (rows, cols)), shape=(n, n))
 
+    @paused_collection
     def numeric(self, parameters: dict[str, float] | None = None) -> NumericEquations:
         """Numeric matrices of the implicit form at the given parameter values.
 
@@ -552,6 +550,7 @@ class Formulation:
                 F[np.ix_(rows, rows)] = matrix
         return F
 
+    @paused_collection
     def symbolic(self) -> SymbolicEquations:
         """Symbolic (sympy) matrices of the implicit form and of the outputs."""
         self._require_linear()
@@ -592,6 +591,7 @@ class Formulation:
                 + "); use Formulation.nonlinear() for the explicit form"
             )
 
+    @paused_collection
     def nonlinear(self):
         """Sympy expressions of the state rates and outputs (see :mod:`bondgraph.nonlinear`)."""
         from .nonlinear import NonlinearEquations
@@ -691,63 +691,98 @@ def _inverse(matrix: sympy.Matrix, name: str) -> sympy.Matrix:
 
 
 # ---------------------------------------------------------------------- evaluation order
-def _evaluation_order(equations: dict[Var, list[_Term]], dependencies: Callable[[Var], list[Var]]) -> list[list[Var]]:
-    """Strongly connected components of the dependency graph, dependencies first (iterative Tarjan)."""
-    index: dict[Var, int] = {}
-    low: dict[Var, int] = {}
-    on_stack: set[Var] = set()
-    stack: list[Var] = []
+def _evaluation_order(equations: dict[Var, list[_Term]], dependencies: dict[Var, list[Var]]) -> list[list[Var]]:
+    """Strongly connected components of the dependency graph, dependencies first.
+
+    The components come from :func:`scipy.sparse.csgraph.connected_components` (Pearce's
+    algorithm, in C), which numbers them in the order it completes them: a component after every
+    component it depends on. That order is checked on every dependency edge; should it not hold,
+    the components are put in order by :func:`_dependency_first_labels`.
+    """
+    from scipy.sparse import csr_array
+    from scipy.sparse.csgraph import connected_components
+
+    variables = list(equations)
+    position = {var: i for i, var in enumerate(variables)}
+    rows: list[int] = []
+    cols: list[int] = []
+    for i, var in enumerate(variables):
+        for dependency in dependencies[var]:
+            j = position.get(dependency)
+            if j is None:  # pragma: no cover - causality guarantees every variable is defined
+                raise EquationError(f"internal error: no equation defines {dependency}")
+            rows.append(i)
+            cols.append(j)
+    n = len(variables)
+    if n == 0:
+        return []
+    tails, heads = np.array(rows, dtype=np.int64), np.array(cols, dtype=np.int64)
+    graph = csr_array((np.ones(len(rows), dtype=np.int8), (tails, heads)), shape=(n, n))
+    count, labels = connected_components(graph, directed=True, connection="strong")
+    if not np.all(labels[heads] <= labels[tails]):
+        labels = _dependency_first_labels(count, labels, tails, heads)
+    ranked = np.argsort(labels, kind="stable")
+    sorted_labels = labels[ranked].tolist()
+    ranked_vars = [variables[k] for k in ranked.tolist()]
     order: list[list[Var]] = []
-    counter = 0
-    missing = None
-    for root in equations:
-        if root in index:
-            continue
-        work = [(root, iter(dependencies(root)))]
-        index[root] = low[root] = counter
-        counter += 1
-        stack.append(root)
-        on_stack.add(root)
-        while work:
-            node, children = work[-1]
-            advanced = False
-            for child in children:
-                if child not in equations:
-                    missing = child
-                    continue
-                if child not in index:
-                    index[child] = low[child] = counter
-                    counter += 1
-                    stack.append(child)
-                    on_stack.add(child)
-                    work.append((child, iter(dependencies(child))))
-                    advanced = True
-                    break
-                if child in on_stack:
-                    low[node] = min(low[node], index[child])
-            if advanced:
-                continue
-            work.pop()
-            if work:
-                parent = work[-1][0]
-                low[parent] = min(low[parent], low[node])
-            if low[node] == index[node]:
-                block = []
-                while True:
-                    v = stack.pop()
-                    on_stack.discard(v)
-                    block.append(v)
-                    if v == node:
-                        break
-                order.append(block)
-    if missing is not None:  # pragma: no cover - causality guarantees every variable is defined
-        raise EquationError(f"internal error: no equation defines {missing}")
+    start = 0
+    for k in range(1, n + 1):
+        if k == n or sorted_labels[k] != sorted_labels[start]:
+            order.append(ranked_vars[start:k])
+            start = k
     return order
+
+
+def _dependency_first_labels(count: int, labels: np.ndarray, tails: np.ndarray, heads: np.ndarray) -> np.ndarray:
+    """Renumber components so that every component comes after those it depends on (Kahn).
+
+    ``tails[i]`` depends on ``heads[i]``; ``labels`` are component numbers in any order.
+    """
+    between = labels[tails] != labels[heads]
+    user, used = labels[tails[between]], labels[heads[between]]
+    edges = set(zip(used.tolist(), user.tolist()))  # used → user, once per pair of components
+    users: list[list[int]] = [[] for _ in range(count)]
+    waiting = [0] * count
+    for a, b in edges:
+        users[a].append(b)
+        waiting[b] += 1
+    ready = [c for c in range(count) if waiting[c] == 0]
+    rank = np.empty(count, dtype=np.int64)
+    done = 0
+    while ready:
+        c = ready.pop()
+        rank[c] = done
+        done += 1
+        for b in users[c]:
+            waiting[b] -= 1
+            if waiting[b] == 0:
+                ready.append(b)
+    if done != count:  # pragma: no cover - components of a graph always form a DAG
+        raise EquationError("internal error: the condensed dependency graph has a cycle")
+    return rank[labels]
 
 
 # ---------------------------------------------------------------------- algebras
 class _Algebra:
     """How values are represented during the walk (see the subclasses)."""
+
+    def combine(self, terms: list[_Term], values: dict[Var, Any], formulation: Formulation):
+        """The value of a defining equation: the sum of its terms."""
+        total = self.zero()
+        for t in terms:
+            if t.kind == "nonlinear":
+                total = self.add(total, self.expression(t.coefficient, values, formulation))
+                continue
+            if t.kind == "var":
+                source = values[t.ref]
+            elif t.kind == "basis":
+                source = self.basis(t.ref)
+            elif t.kind == "dvar":
+                source = self.derivative(values[t.ref], t.ref, formulation)
+            else:  # pragma: no cover - the term kinds are fixed
+                raise AssertionError(t.kind)
+            total = self.add(total, self.scale(source, self.coefficient(t.coefficient, values, formulation)))
+        return total
 
 
 class _LinearAlgebra(_Algebra):
@@ -758,6 +793,31 @@ class _LinearAlgebra(_Algebra):
 
     def basis(self, key: Key):
         return {key: self.one()}
+
+    def combine(self, terms: list[_Term], values: dict[Var, Any], formulation: Formulation) -> dict:
+        """Sum of the terms as one linear combination, built in place (the hot loop of the walk)."""
+        total: dict = {}
+        coefficient = self.coefficient
+        for t in terms:
+            kind = t.kind
+            c = coefficient(t.coefficient, values, formulation)
+            if kind == "basis":
+                key = t.ref
+                total[key] = total[key] + c if key in total else c
+                continue
+            if kind == "var":
+                source = values[t.ref]
+            elif kind == "dvar":
+                source = self.derivative(values[t.ref], t.ref, formulation)
+            else:  # pragma: no cover - linear algebras run only on linear graphs
+                raise AssertionError(kind)
+            if c == 1:
+                for key, v in source.items():
+                    total[key] = total[key] + v if key in total else v
+            else:
+                for key, v in source.items():
+                    total[key] = total[key] + c * v if key in total else c * v
+        return total
 
     def add(self, a: dict, b: dict) -> dict:
         if not a:

@@ -19,6 +19,7 @@ import numpy as np
 from scipy import sparse
 from scipy.sparse import linalg as splinalg
 
+from .collection import paused_collection
 from .equations import Formulation, NumericEquations
 from .errors import ExportError
 from .graph import BondGraph
@@ -53,6 +54,7 @@ class LinearModel:
     shift: np.ndarray | None = None
 
     @classmethod
+    @paused_collection
     def from_equations(cls, equations: NumericEquations) -> LinearModel:
         """Eliminate ``[A]`` and the ``u̇`` term from numeric implicit equations.
 

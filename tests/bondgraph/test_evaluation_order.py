@@ -1,0 +1,105 @@
+"""The causal evaluation order: components of the dependency graph, each after what it uses.
+
+Checked against networkx's strongly connected components (an independent implementation) on
+random dependency graphs, for both the scipy path and the Kahn renumbering it falls back on.
+"""
+
+from __future__ import annotations
+
+import gc
+import random
+
+import networkx as nx
+import numpy as np
+import pytest
+
+from bondgraph import BondGraph
+from bondgraph.collection import paused_collection
+from bondgraph.equations import _dependency_first_labels, _evaluation_order
+
+
+def random_dependencies(seed: int, n: int, edges: int) -> dict:
+    rng = random.Random(seed)
+    variables = [("e" if i % 2 else "f", i) for i in range(n)]
+    deps = {v: [] for v in variables}
+    for _ in range(edges):
+        a, b = rng.choice(variables), rng.choice(variables)
+        deps[a].append(b)
+    return deps
+
+
+def check_order(order: list, deps: dict) -> None:
+    reference = nx.DiGraph()
+    reference.add_nodes_from(deps)
+    reference.add_edges_from((v, d) for v, ds in deps.items() for d in ds)
+    expected = {frozenset(c) for c in nx.strongly_connected_components(reference)}
+    assert {frozenset(block) for block in order} == expected
+    rank = {v: i for i, block in enumerate(order) for v in block}
+    for v, ds in deps.items():
+        for d in ds:
+            assert rank[d] <= rank[v], f"{v} is evaluated before its dependency {d}"
+
+
+@pytest.mark.parametrize("seed, n, edges", [(0, 1, 0), (1, 2, 2), (2, 10, 12), (3, 50, 40), (4, 200, 260), (5, 300, 900)])
+def test_components_in_dependency_order(seed, n, edges):
+    deps = random_dependencies(seed, n, edges)
+    check_order(_evaluation_order(dict.fromkeys(deps), deps), deps)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_kahn_renumbering_puts_shuffled_components_in_order(seed):
+    deps = random_dependencies(seed, 120, 150)
+    variables = list(deps)
+    index = {v: i for i, v in enumerate(variables)}
+    graph = nx.DiGraph()
+    graph.add_nodes_from(range(len(variables)))
+    graph.add_edges_from((index[v], index[d]) for v, ds in deps.items() for d in ds)
+    components = list(nx.strongly_connected_components(graph))
+    random.Random(seed).shuffle(components)  # labels in no particular order
+    labels = np.empty(len(variables), dtype=np.int64)
+    for c, members in enumerate(components):
+        labels[list(members)] = c
+    tails = np.array([index[v] for v, ds in deps.items() for _ in ds], dtype=np.int64)
+    heads = np.array([index[d] for ds in deps.values() for d in ds], dtype=np.int64)
+    ranked = _dependency_first_labels(len(components), labels, tails, heads)
+    assert np.all(ranked[heads] <= ranked[tails])
+    assert len(set(ranked.tolist())) == len(components)
+
+
+def test_collector_is_paused_inside_and_restored_after():
+    seen = []
+
+    @paused_collection
+    def stage(fail: bool):
+        seen.append(gc.isenabled())
+        if fail:
+            raise ValueError("boom")
+
+    was = gc.isenabled()
+    try:
+        gc.enable()
+        stage(False)
+        with pytest.raises(ValueError):
+            stage(True)
+        assert gc.isenabled()
+        gc.disable()  # a caller that paused it keeps it paused
+        stage(False)
+        assert not gc.isenabled()
+    finally:
+        (gc.enable if was else gc.disable)()
+    assert seen == [False, False, False]
+
+
+def test_networkx_view_follows_the_graph():
+    g = BondGraph("view")
+    g.add("F", "Se", input="F")
+    g.add("j", "1")
+    g.connect("F", "j")
+    assert sorted(g.nx.nodes) == ["F", "j"] and g.nx.number_of_edges() == 1
+    g.add("m", "I", inertia=1.0)
+    bond = g.connect("j", "m")
+    view = g.nx
+    assert sorted(view.nodes) == ["F", "j", "m"]
+    assert view.edges["j", "m", bond.id]["bond"] is bond
+    assert view.nodes["m"]["element"] is g.elements["m"]
+    assert g.find_bond(("m", "j")) is bond  # either order, found without the view
