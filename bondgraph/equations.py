@@ -28,6 +28,9 @@ each 1-junction whose displacement is used as a signal or output.
 
 from __future__ import annotations
 
+import itertools
+import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -133,6 +136,7 @@ class Formulation:
         else:
             self._deps = {var: [t.ref for t in terms if t.kind == "var" or t.kind == "dvar"] for var, terms in self._equations.items()}
         self._order = _evaluation_order(self._equations, self._deps)
+        self._loop_plans: dict[int, tuple[list[Var], list[Var]]] = {}  # block index → tearing, on first use
         self._table: _CoefficientTable | None = None
 
     # ------------------------------------------------------------------ states and signals
@@ -425,11 +429,15 @@ class Formulation:
 
         deps = self._deps
         equations = self._equations
-        for block in self._order:
+        plans = self._loop_plans
+        for i, block in enumerate(self._order):
             if len(block) == 1 and block[0] not in deps[block[0]]:
                 values[block[0]] = algebra.combine(equations[block[0]], values, self)
             else:
-                values.update(algebra.solve_loop(block, equations, values, evaluate, self))
+                plan = plans.get(i)
+                if plan is None:
+                    plan = plans[i] = _tearing(block, deps)
+                values.update(algebra.solve_loop(block, plan, equations, values, evaluate, self))
         rates = [evaluate(terms) for terms in self._rates]
         return values, rates
 
@@ -639,9 +647,12 @@ class _CoefficientTable:
     """
 
     def __init__(self, formulation: Formulation) -> None:
-        expressions: set[sympy.Expr] = set()
-        for terms in list(formulation._equations.values()) + list(formulation._rates):
-            expressions.update(t.coefficient for t in terms if t.kind != "nonlinear")
+        distinct: dict[int, sympy.Expr] = {}  # by identity first: terms share few coefficient objects
+        for terms in itertools.chain(formulation._equations.values(), formulation._rates):
+            for t in terms:
+                if t.kind != "nonlinear":
+                    distinct[id(t.coefficient)] = t.coefficient
+        expressions: set[sympy.Expr] = set(distinct.values())
         for e in formulation.graph.elements.values():
             if isinstance(e.value, sympy.MatrixBase):
                 expressions.update(e.value)
@@ -762,6 +773,71 @@ def _dependency_first_labels(count: int, labels: np.ndarray, tails: np.ndarray, 
     return rank[labels]
 
 
+def _tearing(block: list[Var], dependencies: dict[Var, list[Var]]) -> tuple[list[Var], list[Var]]:
+    """Tear variables of an algebraic-loop block, and the order of the others.
+
+    Greedy: variables whose in-block dependencies are all known follow in order; when none is
+    ready, the unknown variable used by the most unknown variables is torn (made an unknown of
+    the small system). A loop through junctions and resistors usually needs one tear whatever
+    the number of bonds around it.
+
+    Returns
+    -------
+    tears : list of Var
+    order : list of Var
+        The other variables, each after everything in the block it depends on.
+    """
+    inside = set(block)
+    users: dict[Var, list[Var]] = {var: [] for var in block}
+    waiting: dict[Var, int] = {}
+    for var in block:
+        used = {d for d in dependencies[var] if d in inside}
+        waiting[var] = len(used)
+        for d in used:
+            users[d].append(var)
+    known: set[Var] = set()
+    ready = [var for var in block if not waiting[var]]
+    tears: list[Var] = []
+    order: list[Var] = []
+    while len(known) < len(block):
+        if ready:
+            var = ready.pop()
+            if var in known:
+                continue
+            order.append(var)
+        else:
+            best = -1
+            for candidate in block:
+                if candidate not in known:
+                    score = sum(1 for u in users[candidate] if u not in known)
+                    if score > best:
+                        var, best = candidate, score
+            tears.append(var)
+        known.add(var)
+        for user in users[var]:
+            waiting[user] -= 1
+            if not waiting[user] and user not in known:
+                ready.append(user)
+    return tears, order
+
+
+def _condition_number(matrix: np.ndarray) -> float:
+    """2-norm condition number of a square matrix (``inf`` when singular).
+
+    Closed form for 2×2 (from ``σ₁σ₂ = |det|`` and ``σ₁² + σ₂² = ‖M‖_F²``), else
+    :func:`numpy.linalg.cond`.
+    """
+    if matrix.shape[0] == 2:
+        (a, b), (c, d) = matrix.tolist()
+        det = abs(a * d - b * c)
+        frobenius2 = a * a + b * b + c * c + d * d
+        if det == 0 or not np.isfinite(frobenius2):
+            return np.inf
+        root = np.sqrt(max(frobenius2 * frobenius2 - 4 * det * det, 0.0))
+        return (frobenius2 + root) / (2 * det)
+    return float(np.linalg.cond(matrix))
+
+
 # ---------------------------------------------------------------------- algebras
 class _Algebra:
     """How values are represented during the walk (see the subclasses)."""
@@ -847,39 +923,85 @@ class _LinearAlgebra(_Algebra):
             out[("d" + kind, i)] = v
         return out
 
-    def solve_loop(self, block, equations, values, evaluate, formulation):
-        """Solve ``v = A v + r`` for the loop variables ``v`` of one block."""
-        position = {v: i for i, v in enumerate(block)}
-        n = len(block)
-        coupling = self.matrix(n, n)
-        rest = []
-        for i, var in enumerate(block):
-            outside = []
+    def solve_loop(self, block, plan, equations, values, evaluate, formulation):
+        """Solve one algebraic-loop block by tearing.
+
+        ``plan = (tears, order)`` (see :func:`_tearing`): each tear variable gets an unknown
+        ``("tear", j)``, the other variables of the block follow from the tears in ``order``, and
+        the tears' own equations give the small system ``t = A t + r``, solved by
+        :meth:`solve_block`; the solution is substituted back.
+        """
+        tears, order = plan
+        inside = set(block)
+        for var in block:
             for t in equations[var]:
-                if t.kind == "var" and t.ref in position:
-                    coupling[i, position[t.ref]] = coupling[i, position[t.ref]] + self.coefficient(t.coefficient, values, formulation)
-                elif t.kind == "nonlinear" or t.kind == "dvar" and t.ref in position:
+                if t.kind == "nonlinear" or t.kind == "dvar" and t.ref in inside:
                     raise EquationError(
                         f"algebraic loop through {', '.join(formulation.loop_elements(block))} is not linear; it cannot be solved"
                     )
-                else:
-                    outside.append(t)
-            rest.append(evaluate(outside))
-        return dict(zip(block, self.solve_block(coupling, rest, formulation.loop_elements(block))))
+        one = self.one()
+        local = dict(values) if len(values) < 64 else _Overlay(values)
+        unknown = [("tear", j) for j in range(len(tears))]
+        for var, key in zip(tears, unknown):
+            local[var] = {key: one}
+        for var in order:
+            local[var] = self.combine(equations[var], local, formulation)
+        n = len(tears)
+        coupling = self.matrix(n, n)
+        rest = []
+        for i, var in enumerate(tears):
+            residual = self.combine(equations[var], local, formulation)
+            for j, key in enumerate(unknown):
+                if key in residual:
+                    coupling[i, j] = residual.pop(key)
+            rest.append(residual)
+        solution = dict(zip(tears, self.solve_block(coupling, rest, lambda: formulation.loop_elements(block))))
+        for var in order:
+            value = local[var]
+            combined = {k: v for k, v in value.items() if k[0] != "tear"}
+            for key, var_t in zip(unknown, tears):
+                c = value.get(key)
+                if c is not None:
+                    for k, v in solution[var_t].items():
+                        combined[k] = combined[k] + c * v if k in combined else c * v
+            solution[var] = combined
+        return solution
+
+
+class _Overlay(dict):
+    """Loop-local values on top of the walk's values, without copying them."""
+
+    def __init__(self, base: dict) -> None:
+        super().__init__()
+        self.base = base
+
+    def __missing__(self, key):
+        return self.base[key]
 
 
 class _NumericAlgebra(_LinearAlgebra):
     def __init__(self, values: dict[sympy.Symbol, float], formulation: Formulation, constants: dict | None = None) -> None:
         self.values = values
         self.cache: dict[sympy.Expr, float] = {}
+        # the same coefficient objects recur in every term: look them up by identity, keeping the
+        # object in the entry so that its id cannot be reused by another expression meanwhile
+        self.by_identity: dict[int, tuple[sympy.Expr, float]] = {}
         for expr, value in (constants or {}).items():
-            if np.isfinite(value):
+            if math.isfinite(value):
                 self.cache[expr] = value
 
     def one(self):
         return 1.0
 
     def coefficient(self, expr: sympy.Expr, values, formulation) -> float:
+        entry = self.by_identity.get(id(expr))
+        if entry is not None and entry[0] is expr:
+            return entry[1]
+        value = self._coefficient(expr)
+        self.by_identity[id(expr)] = (expr, value)
+        return value
+
+    def _coefficient(self, expr: sympy.Expr) -> float:
         cached = self.cache.get(expr)
         if cached is None:
             if expr.is_Number:
@@ -913,10 +1035,17 @@ class _NumericAlgebra(_LinearAlgebra):
 
         if not entries:
             return sparse.csr_array(shape)
-        (rows, cols), data = zip(*entries.keys()), list(entries.values())
-        return sparse.csr_array((np.array(data, dtype=float), (np.array(rows), np.array(cols))), shape=shape)
+        count = len(entries)
+        index = np.fromiter(itertools.chain.from_iterable(entries), dtype=np.int64, count=2 * count).reshape(count, 2)
+        data = np.fromiter(entries.values(), dtype=float, count=count)
+        return sparse.csr_array((data, (index[:, 0], index[:, 1])), shape=shape)
 
-    def solve_block(self, coupling, rest, names):
+    def solve_block(self, coupling, rest, names: Callable[[], list[str]]):
+        """Solve ``(I - coupling) v = rest``; ``names()`` names the loop's elements for an error.
+
+        Blocks of one or two variables (a resistor loop is usually one of these) are solved in
+        closed form; the 2-norm condition number decides singularity, as for larger blocks.
+        """
         n = len(rest)
         keys = sorted({k for r in rest for k in r})
         rhs = np.zeros((n, len(keys)))
@@ -925,18 +1054,21 @@ class _NumericAlgebra(_LinearAlgebra):
             for k, v in r.items():
                 rhs[i, column[k]] = v
         matrix = np.eye(n) - coupling
-        singular = EquationError(
-            f"algebraic loop through {', '.join(names)} has no unique solution (singular); "
-            "change a resistance or add a storage to break the loop"
-        )
-        if n == 1:  # the common case (two resistors): closed form, no LAPACK call
-            scale = max(1.0, abs(coupling[0, 0]))
-            if abs(matrix[0, 0]) <= 1e-14 * scale:
-                raise singular
-            solution = rhs / matrix[0, 0]
+        if n == 1:  # 1 - c cancels when the loop gain c is near one
+            singular = abs(matrix[0, 0]) <= 1e-14 * max(1.0, abs(coupling[0, 0]))
         else:
-            if np.linalg.cond(matrix) > 1e14:
-                raise singular
+            singular = _condition_number(matrix) > 1e14
+        if singular:
+            raise EquationError(
+                f"algebraic loop through {', '.join(names())} has no unique solution (singular); "
+                "change a resistance or add a storage to break the loop"
+            )
+        if n == 1:
+            solution = rhs / matrix[0, 0]
+        elif n == 2:  # Cramer's rule
+            (a, b), (c, d) = matrix
+            solution = np.array([[d, -b], [-c, a]]) @ rhs / (a * d - b * c)
+        else:
             solution = np.linalg.solve(matrix, rhs)
         return [{k: solution[i, j] for k, j in column.items() if solution[i, j] != 0.0} for i in range(n)]
 
@@ -977,7 +1109,7 @@ class _SymbolicAlgebra(_LinearAlgebra):
             out[i, j] = v
         return out
 
-    def solve_block(self, coupling, rest, names):
+    def solve_block(self, coupling, rest, names: Callable[[], list[str]]):
         n = len(rest)
         keys = sorted({k for r in rest for k in r})
         rhs = sympy.zeros(n, len(keys))
@@ -988,7 +1120,7 @@ class _SymbolicAlgebra(_LinearAlgebra):
         det = matrix.det()
         if self._identically_zero(det):
             raise EquationError(
-                f"algebraic loop through {', '.join(names)} has no unique solution (singular); "
+                f"algebraic loop through {', '.join(names())} has no unique solution (singular); "
                 "change a resistance or add a storage to break the loop"
             )
         solution = rhs / det if n == 1 else matrix.LUsolve(rhs)
@@ -1067,26 +1199,13 @@ class _ExpressionAlgebra(_Algebra):
                 out += sympy.diff(a, u) * du
         return out
 
-    def solve_loop(self, block, equations, values, evaluate, formulation):
+    def solve_loop(self, block, plan, equations, values, evaluate, formulation):
         unknowns = [sympy.Dummy(f"{k}{b}") for k, b in block]
         trial = dict(values)
         trial.update(zip(block, unknowns))
         residuals = []
         for var, unknown in zip(block, unknowns):
-            terms = equations[var]
-            total = sympy.Integer(0)
-            for t in terms:
-                if t.kind == "var":
-                    value = trial[t.ref]
-                elif t.kind == "basis":
-                    value = self.basis(t.ref)
-                elif t.kind == "dvar":
-                    value = self.derivative(trial[t.ref], t.ref, formulation)
-                else:
-                    total += self.expression(t.coefficient, trial, formulation)
-                    continue
-                total += value * self.coefficient(t.coefficient, trial, formulation)
-            residuals.append(unknown - total)
+            residuals.append(unknown - self.combine(equations[var], trial, formulation))
         names = ", ".join(formulation.loop_elements(block))
         try:
             matrix, rhs = sympy.linear_eq_to_matrix(residuals, unknowns)

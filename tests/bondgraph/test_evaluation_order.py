@@ -103,3 +103,20 @@ def test_networkx_view_follows_the_graph():
     assert view.edges["j", "m", bond.id]["bond"] is bond
     assert view.nodes["m"]["element"] is g.elements["m"]
     assert g.find_bond(("m", "j")) is bond  # either order, found without the view
+
+
+@pytest.mark.parametrize(
+    "matrix",
+    [[[1.0, 0.0], [0.0, 1.0]], [[2.0, 1.0], [1.0, 3.0]], [[1.0, 1e8], [0.0, 1.0]], [[1.0, 2.0], [2.0, 4.0 + 1e-15]],
+     [[0.0, 1.0], [-1.0, 0.0]], [[1.0, 2.0], [2.0, 4.0]]],
+)
+def test_closed_form_condition_number_matches_numpy(matrix):
+    from bondgraph.equations import _condition_number
+
+    matrix = np.array(matrix)
+    expected = np.linalg.cond(matrix)
+    got = _condition_number(matrix)
+    if expected > 1e14:
+        assert got > 1e14
+    else:
+        assert got == pytest.approx(expected, rel=1e-9)

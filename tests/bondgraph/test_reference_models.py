@@ -264,6 +264,49 @@ def test_algebraic_loop_of_two_resistors_is_solved(R1, R2, R3, L):
     np.testing.assert_allclose(np.array(symbolic.B.subs(values), dtype=float), Formulation(g).numeric().B, rtol=1e-12)
 
 
+def resistor_ladder(series: list[float], shunt: list[float], r_end: float, inductance: float):
+    """Source → N sections (series resistor, shunt resistor to ground) → resistor + inductor."""
+    n = len(series)
+    parameters = {f"a{k}": a for k, a in enumerate(series)} | {f"b{k}": b for k, b in enumerate(shunt)}
+    parameters |= {"R_end": r_end, "L": inductance}
+    elements = [("V", "Se", {"input": "V"})]
+    bonds = []
+    previous = "V"
+    for k in range(n):
+        elements += [(f"s{k}", "1", {}), (f"ra{k}", "R", {"resistance": f"a{k}"}),
+                     (f"n{k}", "0", {}), (f"rb{k}", "R", {"resistance": f"b{k}"})]
+        bonds += [(previous, f"s{k}"), (f"s{k}", f"ra{k}"), (f"s{k}", f"n{k}"), (f"n{k}", f"rb{k}")]
+        previous = f"n{k}"
+    elements += [("end", "1", {}), ("r_end", "R", {"resistance": "R_end"}), ("l", "I", {"inertia": "L"})]
+    bonds += [(previous, "end"), ("end", "r_end"), ("end", "l")]
+    return build("ladder", parameters, elements, bonds, {"i": ("flow", ("end", "l"))})
+
+
+@pytest.mark.parametrize("sections, seed", [(1, 0), (2, 1), (3, 2), (5, 3), (12, 4)])
+def test_resistor_ladder_loops_match_thevenin_reduction(sections, seed):
+    """Several coupled resistor loops (solved by tearing) against the Thévenin equivalent by hand."""
+    rng = np.random.default_rng(seed)
+    series, shunt = rng.uniform(0.5, 5.0, sections), rng.uniform(0.5, 5.0, sections)
+    r_end, inductance = 0.7, 0.05
+    thevenin_v, thevenin_r = 1.0, 0.0  # per volt of source
+    for a, b in zip(series, shunt):
+        thevenin_r += a
+        thevenin_v, thevenin_r = thevenin_v * b / (thevenin_r + b), thevenin_r * b / (thevenin_r + b)
+    g = resistor_ladder(list(series), list(shunt), r_end, inductance)
+    model = linear_model(g)
+    assert model.eigenvalues()[0] == pytest.approx(-(thevenin_r + r_end) / inductance, rel=1e-10)
+    steady = model.C @ np.linalg.solve(-model.A, model.B)
+    assert steady[0, 0] == pytest.approx(thevenin_v / (thevenin_r + r_end), rel=1e-10)
+    if sections <= 3:
+        symbolic = Formulation(g).symbolic()
+        numeric = Formulation(g).numeric()
+        values = g.parameter_values()
+        for name in ("A", "B", "Cx", "Du"):
+            np.testing.assert_allclose(
+                np.array(getattr(symbolic, name).subs(values), dtype=float), getattr(numeric, name), rtol=1e-12, atol=1e-14
+            )
+
+
 def test_singular_algebraic_loop_is_reported_by_name():
     g = resistive_loop(R1=2.0, R2=-2.0)
     with pytest.raises(EquationError, match="r1.*r2|r2.*r1"):
