@@ -107,6 +107,9 @@ def assign_causality(graph: BondGraph) -> CausalityAssignment:
     return _Scap(graph).run()
 
 
+_RELAYS = ("0", "1", "TF", "GY", "MTF", "MGY")  # elements that pass causality from bond to bond
+
+
 class _Scap:
     def __init__(self, graph: BondGraph) -> None:
         self.graph = graph
@@ -117,6 +120,7 @@ class _Scap:
         self.kind = {name: e.kind for name, e in graph.elements.items()}
         self.assigned = dict.fromkeys(graph.elements, 0)
         self.sets = dict.fromkeys(graph.elements, 0)  # bonds on which the node sets the effort
+        self.relays = {name for name, kind in self.kind.items() if kind in _RELAYS}  # pass causality on
         self.queue: deque[str] = deque()
         self.current = ""
 
@@ -129,11 +133,10 @@ class _Scap:
             return
         self.setter[bond.id] = setter
         self.origin[bond.id] = self.current
+        self.sets[setter] += 1
         for end in (bond.tail, bond.head):
             self.assigned[end] += 1
-            if end == setter:
-                self.sets[end] += 1
-            if self.kind[end] in ("0", "1", "TF", "GY", "MTF", "MGY"):
+            if end in self.relays:
                 self.queue.append(end)
 
     def conflict(self, bond: Bond, junction: str | None) -> None:
@@ -250,16 +253,17 @@ class _Scap:
         return CausalityAssignment(self.graph, list(self.setter), dependent, loop_resistors, zero_order)
 
     def verify(self) -> None:
-        for name, kind in self.kind.items():
+        """Recount, from the bonds, the junction and two-port rules (a check on the procedure)."""
+        setter = self.setter
+        for name in self.relays:
+            kind = self.kind[name]
             bonds = self.node_bonds[name]
-            sets = sum(1 for b in bonds if self.setter[b.id] == name)
-            ok = {
-                "0": sets == len(bonds) - 1,
-                "1": sets == 1,
-                "TF": sets == 1,
-                "MTF": sets == 1,
-                "GY": sets in (0, 2),
-                "MGY": sets in (0, 2),
-            }.get(kind, True)
+            sets = sum(1 for b in bonds if setter[b.id] == name)
+            if kind == "0":
+                ok = sets == len(bonds) - 1
+            elif kind in ("1", "TF", "MTF"):
+                ok = sets == 1
+            else:  # GY, MGY
+                ok = sets in (0, 2)
             if not ok:
                 raise CausalityError(f"internal check failed: junction rule violated at {kind} {name!r}")
