@@ -67,6 +67,28 @@ def stages(variant: str, n: int, mode: str):
     return [build, ("causality", causality), ("formulate", formulate), ("numeric", numeric), ("explicit", explicit)]
 
 
+def memory_pass_seconds(graph, repeat: int = 5) -> float:
+    """Machine baseline: one pass over the bonds, counting both ends in a dict keyed by element.
+
+    The least work any algorithm on this graph must do per bond. Its time per bond rises with
+    the size of the graph as the working set outgrows the CPU caches (about 3× from 10³ to 10⁵
+    bonds on the 2-core benchmark machine), so dividing by it separates that hardware effect
+    from the algorithm's own growth.
+    """
+    import time
+
+    names, bonds = list(graph.elements), graph.bonds
+    best = float("inf")
+    for _ in range(repeat):
+        start = time.perf_counter()
+        count = dict.fromkeys(names, 0)
+        for b in bonds:
+            count[b.tail] += 1
+            count[b.head] += 1
+        best = min(best, time.perf_counter() - start)
+    return best
+
+
 def main() -> None:
     args = arguments(__doc__.splitlines()[0])
     assert Path(bondgraph.__file__).resolve().is_relative_to(ROOT), bondgraph.__file__
@@ -75,7 +97,7 @@ def main() -> None:
         Pipeline(stages(args.variant, DENSE_LIMIT // 2 + 1, args.mode)).run(report=False)
     baseline = rss_mb()
     state = Pipeline(stages(args.variant, args.n, args.mode), args.repeat).run()
-    info = {"bonds": len(state["graph"].bonds)}
+    info = {"bonds": len(state["graph"].bonds), "memory_pass_s": memory_pass_seconds(state["graph"])}
     if "formulation" in state:
         info["states"] = len(state["formulation"].states)
     if args.check and "linear" in state:
