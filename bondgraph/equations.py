@@ -137,6 +137,7 @@ class Formulation:
             self._deps = {var: [t.ref for t in terms if t.kind == "var" or t.kind == "dvar"] for var, terms in self._equations.items()}
         self._order = _evaluation_order(self._equations, self._deps)
         self._loop_plans: dict[int, tuple[list[Var], list[Var]]] = {}  # block index → tearing, on first use
+        self._tearing_by_shape: dict[tuple, tuple[list[int], list[int]]] = {}  # repeated sub-models tear alike
         self._table: _CoefficientTable | None = None
 
     # ------------------------------------------------------------------ states and signals
@@ -432,14 +433,32 @@ class Formulation:
         plans = self._loop_plans
         for i, block in enumerate(self._order):
             if len(block) == 1 and block[0] not in deps[block[0]]:
-                values[block[0]] = algebra.combine(equations[block[0]], values, self)
+                terms = equations[block[0]]
+                if len(terms) == 1 and terms[0].kind == "var" and terms[0].coefficient is ONE:
+                    values[block[0]] = values[terms[0].ref]  # a junction equality: share the value (never changed in place)
+                else:
+                    values[block[0]] = algebra.combine(terms, values, self)
             else:
                 plan = plans.get(i)
                 if plan is None:
-                    plan = plans[i] = _tearing(block, deps)
+                    plan = plans[i] = self._loop_plan(block)
                 values.update(algebra.solve_loop(block, plan, equations, values, evaluate, self))
         rates = [evaluate(terms) for terms in self._rates]
         return values, rates
+
+    def _loop_plan(self, block: list[Var]) -> tuple[list[Var], list[Var]]:
+        """Tear variables and evaluation order of a loop block (see :func:`_tearing`).
+
+        The tearing is worked out on the block's shape (who uses whom, by position in the block)
+        and kept: the many identical loops of a repeated sub-model are torn once.
+        """
+        position = {var: k for k, var in enumerate(block)}
+        shape = tuple(tuple(sorted({position[d] for d in self._deps[var] if d in position})) for var in block)
+        plan = self._tearing_by_shape.get(shape)
+        if plan is None:
+            plan = self._tearing_by_shape[shape] = _tearing(list(range(len(block))), dict(enumerate(shape)))
+        tears, order = plan
+        return [block[k] for k in tears], [block[k] for k in order]
 
     def loop_elements(self, block: list[Var]) -> list[str]:
         """Names of the elements around the bonds of an algebraic-loop block."""
@@ -773,8 +792,10 @@ def _dependency_first_labels(count: int, labels: np.ndarray, tails: np.ndarray, 
     return rank[labels]
 
 
-def _tearing(block: list[Var], dependencies: dict[Var, list[Var]]) -> tuple[list[Var], list[Var]]:
+def _tearing(block: list, dependencies: dict) -> tuple[list, list]:
     """Tear variables of an algebraic-loop block, and the order of the others.
+
+    ``block`` lists the variables (any hashable labels), ``dependencies[v]`` those ``v`` uses.
 
     Greedy: variables whose in-block dependencies are all known follow in order; when none is
     ready, the unknown variable used by the most unknown variables is torn (made an unknown of

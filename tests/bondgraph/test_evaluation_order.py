@@ -120,3 +120,29 @@ def test_closed_form_condition_number_matches_numpy(matrix):
         assert got > 1e14
     else:
         assert got == pytest.approx(expected, rel=1e-9)
+
+
+@pytest.mark.parametrize("seed, n, edges", [(0, 1, 1), (1, 5, 8), (2, 8, 8), (3, 20, 45), (4, 60, 200)])
+def test_tearing_leaves_every_variable_computable_in_order(seed, n, edges):
+    from bondgraph.equations import _tearing
+
+    deps = random_dependencies(seed, n, edges)
+    for block in _evaluation_order(dict.fromkeys(deps), deps):
+        tears, order = _tearing(block, deps)
+        assert sorted(tears + order) == sorted(block)
+        known = set(tears)
+        for var in order:
+            assert all(d in known for d in deps[var] if d in block), f"{var} evaluated before a dependency"
+            known.add(var)
+        cyclic = len(block) > 1 or block[0] in deps[block[0]]
+        assert bool(tears) == cyclic
+
+
+@pytest.mark.parametrize("n", [1, 2, 8, 50])
+def test_a_simple_cycle_is_torn_once(n):
+    from bondgraph.equations import _tearing
+
+    block = list(range(n))
+    deps = {k: [(k + 1) % n] for k in block}
+    tears, order = _tearing(block, deps)
+    assert len(tears) == 1 and len(order) == n - 1
