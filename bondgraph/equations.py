@@ -138,6 +138,7 @@ class Formulation:
         self._order = _evaluation_order(self._equations, self._deps)
         self._loop_plans: dict[int, tuple[list[Var], list[Var]]] = {}  # block index → tearing, on first use
         self._tearing_by_shape: dict[tuple, tuple[list[int], list[int]]] = {}  # repeated sub-models tear alike
+        self._linear_loops: dict[int, bool] = {}  # id of a block of the evaluation order → linear in itself
         self._table: _CoefficientTable | None = None
 
     # ------------------------------------------------------------------ states and signals
@@ -459,6 +460,18 @@ class Formulation:
             plan = self._tearing_by_shape[shape] = _tearing(list(range(len(block))), dict(enumerate(shape)))
         tears, order = plan
         return [block[k] for k in tears], [block[k] for k in order]
+
+    def linear_loop(self, block: list[Var]) -> bool:
+        """Whether a loop block is linear in its own variables (no nonlinear term, no derivative of
+        a variable of the block), decided once per block."""
+        key = id(block)  # blocks live as long as the formulation's evaluation order
+        known = self._linear_loops.get(key)
+        if known is None:
+            inside = set(block)
+            known = self._linear_loops[key] = not any(
+                t.kind == "nonlinear" or t.kind == "dvar" and t.ref in inside for var in block for t in self._equations[var]
+            )
+        return known
 
     def loop_elements(self, block: list[Var]) -> list[str]:
         """Names of the elements around the bonds of an algebraic-loop block."""
@@ -953,13 +966,10 @@ class _LinearAlgebra(_Algebra):
         :meth:`solve_block`; the solution is substituted back.
         """
         tears, order = plan
-        inside = set(block)
-        for var in block:
-            for t in equations[var]:
-                if t.kind == "nonlinear" or t.kind == "dvar" and t.ref in inside:
-                    raise EquationError(
-                        f"algebraic loop through {', '.join(formulation.loop_elements(block))} is not linear; it cannot be solved"
-                    )
+        if not formulation.linear_loop(block):
+            raise EquationError(
+                f"algebraic loop through {', '.join(formulation.loop_elements(block))} is not linear; it cannot be solved"
+            )
         one = self.one()
         local = dict(values) if len(values) < 64 else _Overlay(values)
         unknown = [("tear", j) for j in range(len(tears))]
