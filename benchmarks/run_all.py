@@ -190,7 +190,9 @@ def ensure_venv(key: str) -> tuple[str | None, str]:
 def repeats(n: int, fast: bool) -> int:
     if not fast:
         return 1
-    return 11 if n <= 50 else 5 if n <= 200 else 1  # small sizes take milliseconds: medians of many, other work on the machine shows
+    # medians: small sizes take milliseconds and other work on the machine shows; the largest
+    # still gets three samples, so one disturbed run cannot make or break a scaling target
+    return 11 if n <= 50 else 5 if n <= 1000 else 3
 
 
 def series(label, python, script, variant, sizes, cap, memory_gb, mode=None, fast=False) -> list[dict]:

@@ -2,9 +2,10 @@
 
 After causality assignment every bond effort and flow is *defined* by exactly one element: the
 one that imposes it. :class:`Formulation` writes those defining equations once (constitutive
-laws, junction sums, TF/GY relations), orders the variables by their dependencies (Tarjan's
-strongly connected components: a component larger than one variable is an algebraic loop and is
-solved as a small linear block), and evaluates every variable as a combination of the states
+laws, junction sums, TF/GY relations), orders the variables by their dependencies (strongly
+connected components, by scipy: a component larger than one variable is an algebraic loop; it is
+torn — a few of its variables become unknowns, the others follow from them in order — and the
+small linear system of the tears is solved), and evaluates every variable as a combination of the states
 ``x``, their rates ``ẋ`` (which appear through dependent storage), the inputs ``u`` and their
 rates ``u̇`` (a flow source driving a dependent inertia). Collecting the state rates gives the
 implicit form

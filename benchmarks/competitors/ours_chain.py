@@ -67,7 +67,7 @@ def stages(variant: str, n: int, mode: str):
     return [build, ("causality", causality), ("formulate", formulate), ("numeric", numeric), ("explicit", explicit)]
 
 
-def memory_pass_seconds(graph, repeat: int = 5) -> float:
+def memory_pass_seconds(graph, repeat: int = 5, budget_s: float = 0.1) -> float:
     """Machine baseline: one pass over the bonds, counting both ends in a dict keyed by element.
 
     The least work any algorithm on this graph must do per bond. Its time per bond rises with
@@ -78,14 +78,15 @@ def memory_pass_seconds(graph, repeat: int = 5) -> float:
     import time
 
     names, bonds = list(graph.elements), graph.bonds
-    best = float("inf")
-    for _ in range(repeat):
+    best, spent, runs = float("inf"), 0.0, 0
+    while runs < repeat or spent < budget_s:  # the minimum of many: a short pass is easily disturbed
         start = time.perf_counter()
         count = dict.fromkeys(names, 0)
         for b in bonds:
             count[b.tail] += 1
             count[b.head] += 1
-        best = min(best, time.perf_counter() - start)
+        elapsed = time.perf_counter() - start
+        best, spent, runs = min(best, elapsed), spent + elapsed, runs + 1
     return best
 
 
