@@ -125,17 +125,20 @@ class Formulation:
         self._signal_terms = {name: self._signal_term(sig) for name, sig in self._signals.items()}
         self._signal_symbol = {graph._symbols[name]: name for name in graph.signals}
         self._make_equations()
-        # only a modulated TF/GY carries signals in its coefficients (model checks keep them out of
-        # every other constitutive value): without one, dependencies are the referenced variables
+        # signals appear in coefficients only through a modulated TF/GY and in the "nonlinear" terms
+        # of modulated sources (model checks keep them out of every other constitutive value):
+        # elsewhere the dependencies are just the referenced variables
         dynamic = set(self._signal_symbol) | set(self._input_symbol)
         self._modulated_coefficients = any(
             e.kind in ("MTF", "MGY") and e.value.free_symbols & dynamic for e in graph.elements.values()
         )
         self.linear = self._is_linear()
-        if self._modulated_coefficients:
-            self._deps = {var: self._dependencies(var) for var in self._equations}
-        else:
-            self._deps = {var: [t.ref for t in terms if t.kind == "var" or t.kind == "dvar"] for var, terms in self._equations.items()}
+        self._deps = {}
+        for var, terms in self._equations.items():
+            if self._modulated_coefficients or any(t.kind == "nonlinear" for t in terms):
+                self._deps[var] = self._dependencies(var)
+            else:
+                self._deps[var] = [t.ref for t in terms if t.kind == "var" or t.kind == "dvar"]
         self._order = _evaluation_order(self._equations, self._deps)
         self._loop_plans: dict[int, tuple[list[Var], list[Var]]] = {}  # block index → tearing, on first use
         self._tearing_by_shape: dict[tuple, tuple[list[int], list[int]]] = {}  # repeated sub-models tear alike

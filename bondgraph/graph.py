@@ -295,7 +295,7 @@ class BondGraph:
     def expression(self, raw: Any, where: str, signals: bool = True) -> sympy.Expr:
         """Parse ``raw`` (number, name, expression string or sympy expression) against this graph."""
         if isinstance(raw, sympy.Basic):
-            unknown = sorted(s.name for s in raw.free_symbols if s.name not in self._symbols)
+            unknown = sorted(str(s) for s in raw.free_symbols if self._symbols.get(s.name) != s)  # this graph's own symbols only
             if unknown:
                 raise ExpressionError(f"{where}: unknown name {unknown[0]!r}; declare it as a parameter first")
             expr = raw

@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import sympy
 from reference_graphs import pendulum
 from scipy.integrate import solve_ivp
 
-from bondgraph import EquationError, Formulation
+from bondgraph import BondGraph, EquationError, Formulation
 
 
 @pytest.mark.parametrize("theta0, c", [(0.3, 0.0), (2.5, 0.0), (1.0, 0.4)])
@@ -87,3 +88,31 @@ def test_parameter_named_like_a_state_does_not_corrupt_the_equations():
     rates = equations.rhs(0.0, x, [0.0])
     m, L = 1.3, 0.8
     assert rates[equations.states.index("disp_joint")] == pytest.approx(0.4 / (m * L**2))
+
+
+def quadratic_drag(own_bond: bool):
+    """A mass under a force and quadratic drag ``-c v²``; the drag reads the mass flow, or (if
+    ``own_bond``) the flow on its own bond, which is the same velocity."""
+    g = BondGraph("drag")
+    g.parameter("m", 2.0)
+    g.parameter("c", 0.3)
+    g.signal("v", "flow", ("drag", "j") if own_bond else ("j", "mass"))
+    g.add("drag", "MSe", value="-c*v**2")
+    g.add("F", "Se", input="F")
+    g.add("j", "1")
+    g.add("mass", "I", inertia="m")
+    g.connect("drag", "j")
+    g.connect("F", "j")
+    g.connect("j", "mass")
+    return g
+
+
+@pytest.mark.parametrize("own_bond", [False, True])
+def test_nonlinear_source_is_evaluated_after_the_signal_it_reads(own_bond):
+    """ṗ = F − c (p/m)², by hand; the source must come after the flow it depends on."""
+    g = quadratic_drag(own_bond)
+    equations = Formulation(g).nonlinear()
+    (rate,) = equations.rates
+    p, F = sympy.Symbol("p_mass", real=True), g.inputs["F"].symbol
+    m, c = g.parameters["m"].symbol, g.parameters["c"].symbol
+    assert sympy.simplify(rate - (F - c * p**2 / m**2)) == 0
