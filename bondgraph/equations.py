@@ -77,6 +77,13 @@ class State:
     port: int | None = None
 
 
+@dataclass(frozen=True, slots=True)
+class _LoopPlan:
+    tears: list  # variables made unknowns of the small system (symbolic evaluation)
+    order: list  # the block's other variables, each after its dependencies in the block
+    linear: bool  # no nonlinear term and no derivative of a variable of the block
+
+
 @dataclass(slots=True)
 class _Term:
     coefficient: sympy.Expr
@@ -140,9 +147,8 @@ class Formulation:
             else:
                 self._deps[var] = [t.ref for t in terms if t.kind == "var" or t.kind == "dvar"]
         self._order = _evaluation_order(self._equations, self._deps)
-        self._loop_plans: dict[int, tuple[list[Var], list[Var]]] = {}  # block index → tearing, on first use
+        self._loop_plans: dict[int, _LoopPlan] = {}  # block index → tearing, on first use
         self._tearing_by_shape: dict[tuple, tuple[list[int], list[int]]] = {}  # repeated sub-models tear alike
-        self._linear_loops: dict[int, bool] = {}  # id of a block of the evaluation order → linear in itself
         self._table: _CoefficientTable | None = None
 
     # ------------------------------------------------------------------ states and signals
@@ -451,31 +457,22 @@ class Formulation:
         rates = [evaluate(terms) for terms in self._rates]
         return values, rates
 
-    def _loop_plan(self, block: list[Var]) -> tuple[list[Var], list[Var]]:
-        """Tear variables and evaluation order of a loop block (see :func:`_tearing`).
+    def _loop_plan(self, block: list[Var]) -> _LoopPlan:
+        """Tearing and linearity of a loop block (see :func:`_tearing`), worked out once.
 
-        The tearing is worked out on the block's shape (who uses whom, by position in the block)
-        and kept: the many identical loops of a repeated sub-model are torn once.
+        The tearing is found on the block's shape (who uses whom, by position in the block) and
+        kept: the many identical loops of a repeated sub-model are torn once.
         """
         position = {var: k for k, var in enumerate(block)}
         shape = tuple(tuple(sorted({position[d] for d in self._deps[var] if d in position})) for var in block)
-        plan = self._tearing_by_shape.get(shape)
-        if plan is None:
-            plan = self._tearing_by_shape[shape] = _tearing(list(range(len(block))), dict(enumerate(shape)))
-        tears, order = plan
-        return [block[k] for k in tears], [block[k] for k in order]
-
-    def linear_loop(self, block: list[Var]) -> bool:
-        """Whether a loop block is linear in its own variables (no nonlinear term, no derivative of
-        a variable of the block), decided once per block."""
-        key = id(block)  # blocks live as long as the formulation's evaluation order
-        known = self._linear_loops.get(key)
-        if known is None:
-            inside = set(block)
-            known = self._linear_loops[key] = not any(
-                t.kind == "nonlinear" or t.kind == "dvar" and t.ref in inside for var in block for t in self._equations[var]
-            )
-        return known
+        torn = self._tearing_by_shape.get(shape)
+        if torn is None:
+            torn = self._tearing_by_shape[shape] = _tearing(list(range(len(block))), dict(enumerate(shape)))
+        linear = not any(
+            t.kind == "nonlinear" or t.kind == "dvar" and t.ref in position for var in block for t in self._equations[var]
+        )
+        tears, order = torn
+        return _LoopPlan([block[k] for k in tears], [block[k] for k in order], linear)
 
     def loop_elements(self, block: list[Var]) -> list[str]:
         """Names of the elements around the bonds of an algebraic-loop block."""
@@ -961,19 +958,39 @@ class _LinearAlgebra(_Algebra):
             out[("d" + kind, i)] = v
         return out
 
-    def solve_loop(self, block, plan, equations, values, evaluate, formulation):
-        """Solve one algebraic-loop block by tearing.
+    tearing = False  # solve loops by tearing (symbolic) or as one pivoted block (numeric)
 
-        ``plan = (tears, order)`` (see :func:`_tearing`): each tear variable gets an unknown
-        ``("tear", j)``, the other variables of the block follow from the tears in ``order``, and
-        the tears' own equations give the small system ``t = A t + r``, solved by
-        :meth:`solve_block`; the solution is substituted back.
-        """
-        tears, order = plan
-        if not formulation.linear_loop(block):
+    def solve_loop(self, block, plan, equations, values, evaluate, formulation):
+        """Solve one algebraic-loop block ``v = C v + r`` (see :meth:`_solve_whole`, :meth:`_solve_torn`)."""
+        if not plan.linear:
             raise EquationError(
                 f"algebraic loop through {', '.join(formulation.loop_elements(block))} is not linear; it cannot be solved"
             )
+        if self.tearing:
+            return self._solve_torn(block, plan, equations, values, formulation)
+        return self._solve_whole(block, equations, values, evaluate, formulation)
+
+    def _solve_whole(self, block, equations, values, evaluate, formulation):
+        """All variables of the block as unknowns: one pivoted solve, accurate whatever the scaling."""
+        position = {v: i for i, v in enumerate(block)}
+        n = len(block)
+        coupling = self.matrix(n, n)
+        rest = []
+        for i, var in enumerate(block):
+            outside = []
+            for t in equations[var]:
+                if t.kind == "var" and t.ref in position:
+                    coupling[i, position[t.ref]] += self.coefficient(t.coefficient, values, formulation)
+                else:
+                    outside.append(t)
+            rest.append(evaluate(outside))
+        return dict(zip(block, self.solve_block(coupling, rest, lambda: formulation.loop_elements(block))))
+
+    def _solve_torn(self, block, plan, equations, values, formulation):
+        """Tearing: each tear variable gets an unknown ``("tear", j)``, the others follow from the
+        tears in order, and the tears' own equations give the small system ``t = A t + r``; the
+        solution is substituted back and every entry simplified (:meth:`finish`)."""
+        tears, order = plan.tears, plan.order
         one = self.one()
         local = dict(values) if len(values) < 64 else _Overlay(values)
         unknown = [("tear", j) for j in range(len(tears))]
@@ -1000,7 +1017,11 @@ class _LinearAlgebra(_Algebra):
                     for k, v in solution[var_t].items():
                         combined[k] = combined[k] + c * v if k in combined else c * v
             solution[var] = combined
-        return solution
+        return {var: self.finish(value) for var, value in solution.items()}
+
+    def finish(self, value: dict) -> dict:
+        """A loop variable's combination as returned from :meth:`_solve_torn`."""
+        return value
 
 
 class _Overlay(dict):
@@ -1078,8 +1099,9 @@ class _NumericAlgebra(_LinearAlgebra):
     def solve_block(self, coupling, rest, names: Callable[[], list[str]]):
         """Solve ``(I - coupling) v = rest``; ``names()`` names the loop's elements for an error.
 
-        Blocks of one or two variables (a resistor loop is usually one of these) are solved in
-        closed form; the 2-norm condition number decides singularity, as for larger blocks.
+        The matrix is equilibrated first (rows, then columns scaled to unit largest entry: a
+        loop mixes efforts and flows, whose sizes differ by the resistances), then its 2-norm
+        condition number decides singularity; 1×1 and 2×2 blocks are solved in closed form.
         """
         n = len(rest)
         keys = sorted({k for r in rest for k in r})
@@ -1089,22 +1111,32 @@ class _NumericAlgebra(_LinearAlgebra):
             for k, v in r.items():
                 rhs[i, column[k]] = v
         matrix = np.eye(n) - coupling
+        singular = EquationError(
+            f"algebraic loop through {', '.join(names())} has no unique solution (singular); "
+            "change a resistance or add a storage to break the loop"
+        )
         if n == 1:  # 1 - c cancels when the loop gain c is near one
-            singular = abs(matrix[0, 0]) <= 1e-14 * max(1.0, abs(coupling[0, 0]))
-        else:
-            singular = _condition_number(matrix) > 1e14
-        if singular:
-            raise EquationError(
-                f"algebraic loop through {', '.join(names())} has no unique solution (singular); "
-                "change a resistance or add a storage to break the loop"
-            )
-        if n == 1:
+            if abs(matrix[0, 0]) <= 1e-14 * max(1.0, abs(coupling[0, 0])):
+                raise singular
             solution = rhs / matrix[0, 0]
-        elif n == 2:  # Cramer's rule
-            (a, b), (c, d) = matrix
-            solution = np.array([[d, -b], [-c, a]]) @ rhs / (a * d - b * c)
         else:
-            solution = np.linalg.solve(matrix, rhs)
+            row_size = np.abs(matrix).max(axis=1)
+            if not np.all(row_size > 0):
+                raise singular
+            scaled = matrix / row_size[:, None]
+            col_size = np.abs(scaled).max(axis=0)
+            if not np.all(col_size > 0):
+                raise singular
+            scaled /= col_size[None, :]
+            if _condition_number(scaled) > 1e14:
+                raise singular
+            scaled_rhs = rhs / row_size[:, None]
+            if n == 2:  # Cramer's rule on the equilibrated matrix
+                (a, b), (c, d) = scaled
+                y = np.array([[d, -b], [-c, a]]) @ scaled_rhs / (a * d - b * c)
+            else:
+                y = np.linalg.solve(scaled, scaled_rhs)
+            solution = y / col_size[:, None]
         return [{k: solution[i, j] for k, j in column.items() if solution[i, j] != 0.0} for i in range(n)]
 
     def evaluate_defaults(self, defaults: dict[str, sympy.Expr]) -> dict[str, float]:
@@ -1142,6 +1174,21 @@ class _SymbolicAlgebra(_LinearAlgebra):
         out = sympy.zeros(*shape)
         for (i, j), v in values.items():
             out[i, j] = v
+        return out
+
+    tearing = True  # few unknowns for sympy: the cost of a loop no longer grows with its length
+
+    def finish(self, value: dict) -> dict:
+        """Each coefficient as one cancelled fraction (``R2/(R1 + R2)``, not ``1 - R1/(R2 (R1/R2 + 1))``):
+        simpler code, and no division by a parameter that may be zero."""
+        cancelled = self.__dict__.setdefault("_cancelled", {})  # repeated loops repeat their coefficients
+        out = {}
+        for key, v in value.items():
+            c = cancelled.get(v)
+            if c is None:
+                c = cancelled[v] = sympy.cancel(v)
+            if c != 0:
+                out[key] = c
         return out
 
     def solve_block(self, coupling, rest, names: Callable[[], list[str]]):

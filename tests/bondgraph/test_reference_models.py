@@ -248,7 +248,11 @@ def resistive_loop(R1=2.0, R2=3.0, R3=0.5, L=0.1):
     )
 
 
-@pytest.mark.parametrize("R1, R2, R3, L", [(2.0, 3.0, 0.5, 0.1), (1.0, 1.0, 0.0, 1.0), (100.0, 0.1, 5.0, 2e-3)])
+@pytest.mark.parametrize(
+    "R1, R2, R3, L",
+    # the last two are well conditioned loops whose efforts and flows differ by 10⁸: equilibrated, not "singular"
+    [(2.0, 3.0, 0.5, 0.1), (1.0, 1.0, 0.0, 1.0), (100.0, 0.1, 5.0, 2e-3), (1e8, 1e8, 0.5, 0.1), (1e-8, 1e-8, 1e-8, 1e-3)],
+)
 def test_algebraic_loop_of_two_resistors_is_solved(R1, R2, R3, L):
     g = resistive_loop(R1, R2, R3, L)
     causality = assign_causality(g)
@@ -305,6 +309,15 @@ def test_resistor_ladder_loops_match_thevenin_reduction(sections, seed):
             np.testing.assert_allclose(
                 np.array(getattr(symbolic, name).subs(values), dtype=float), getattr(numeric, name), rtol=1e-12, atol=1e-14
             )
+
+
+def test_symbolic_loop_solution_is_one_fraction_defined_at_a_zero_resistance():
+    """R2/(R1 + R2), not 1 - R1/(R2 (R1/R2 + 1)): the generated code must not divide by R2."""
+    g = resistive_loop()
+    symbolic = Formulation(g).symbolic()
+    R1, R2 = g.parameters["R1"].symbol, g.parameters["R2"].symbol
+    assert symbolic.E[0, 0].subs(R2, 0) == 0
+    assert symbolic.E[0, 0].subs(R1, 0) == 1
 
 
 def test_singular_algebraic_loop_is_reported_by_name():
