@@ -255,8 +255,9 @@ class _Scap:
     def verify(self) -> None:
         """Recount, from the bonds, the junction and two-port rules (a check on the procedure)."""
         setter = self.setter
-        for name in self.relays:
-            kind = self.kind[name]
+        for name, kind in self.kind.items():  # in element order: the first violation is reported
+            if name not in self.relays:
+                continue
             bonds = self.node_bonds[name]
             sets = sum(1 for b in bonds if setter[b.id] == name)
             if kind == "0":

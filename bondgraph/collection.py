@@ -8,6 +8,9 @@ time of those stages without finding anything to collect: these stages make no r
 of their own. :func:`paused_collection` switches the collector off for the duration of one stage
 and restores the caller's setting afterwards (nesting is safe); reference counting still frees
 everything as usual.
+
+The collector's switch is process-wide: a stage running while another thread toggles it, or two
+stages in two threads, can leave the collector on for part of a stage (never off for good).
 """
 
 from __future__ import annotations

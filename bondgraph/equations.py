@@ -761,7 +761,7 @@ def _evaluation_order(equations: dict[Var, list[_Term]], dependencies: dict[Var,
     if n == 0:
         return []
     tails, heads = np.array(rows, dtype=np.int64), np.array(cols, dtype=np.int64)
-    graph = csr_array((np.ones(len(rows), dtype=np.int8), (tails, heads)), shape=(n, n))
+    graph = csr_array((np.ones(len(rows), dtype=np.int32), (tails, heads)), shape=(n, n))  # duplicates sum
     count, labels = connected_components(graph, directed=True, connection="strong")
     if not np.all(labels[heads] <= labels[tails]):
         labels = _dependency_first_labels(count, labels, tails, heads)
@@ -809,7 +809,9 @@ def _dependency_first_labels(count: int, labels: np.ndarray, tails: np.ndarray, 
 def _tearing(block: list, dependencies: dict) -> tuple[list, list]:
     """Tear variables of an algebraic-loop block, and the order of the others.
 
-    ``block`` lists the variables (any hashable labels), ``dependencies[v]`` those ``v`` uses.
+    ``block`` lists the variables, ``dependencies[v]`` those ``v`` uses. The result depends on
+    set iteration order, so pass integer labels (as :meth:`Formulation._loop_plan` does) for a
+    tearing that is the same under every ``PYTHONHASHSEED``.
 
     Greedy: variables whose in-block dependencies are all known follow in order; when none is
     ready, the unknown variable used by the most unknown variables is torn (made an unknown of
@@ -1025,7 +1027,11 @@ class _LinearAlgebra(_Algebra):
 
 
 class _Overlay(dict):
-    """Loop-local values on top of the walk's values, without copying them."""
+    """Loop-local values on top of the walk's values, without copying them.
+
+    Only ``overlay[key]`` reaches the base values (``__missing__``); ``get`` and ``in`` see the
+    local ones alone.
+    """
 
     def __init__(self, base: dict) -> None:
         super().__init__()

@@ -123,7 +123,8 @@ class BondGraph:
         """The graph as a networkx ``MultiDiGraph`` (nodes: element names with attribute
         ``element``; edges tail → head keyed by bond id with attribute ``bond``).
 
-        Built on first use after a change; treat it as a read-only view.
+        Built on first use after a change: a snapshot, so read ``graph.nx`` again after adding
+        elements or bonds, and do not edit it (edits are not seen by the bond graph).
         """
         graph = self._nx
         if graph is None or graph.number_of_nodes() != len(self.elements) or graph.number_of_edges() != len(self._bonds):
