@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from reference_graphs import build
+from reference_graphs import QUARTER_CAR, build, quarter_car, resistive_loop, rlc
 
 from bondgraph import BondGraph, EquationError, ExportError, Formulation, assign_causality, linear_model
 from bondgraph.library import mass, spring_damper
@@ -25,15 +25,6 @@ def first_order(M: np.ndarray, C: np.ndarray, K: np.ndarray) -> np.ndarray:
 
 
 # ---------------------------------------------------------------------------------------- RLC
-def rlc(R=2.0, L=0.5, C=1e-2):
-    return build(
-        "rlc",
-        {"R": R, "L": L, "Cap": C},
-        [("V", "Se", {"input": "V"}), ("loop", "1", {}), ("r", "R", {"resistance": "R"}),
-         ("l", "I", {"inertia": "L"}), ("c", "C", {"compliance": "Cap"})],
-        [("V", "loop"), ("loop", "r"), ("loop", "l"), ("loop", "c")],
-        {"i": ("flow", ("loop", "l")), "v_c": ("effort", ("loop", "c"))},
-    )
 
 
 @pytest.mark.parametrize("R, L, C", [(2.0, 0.5, 1e-2), (10.0, 1e-3, 1e-6), (0.1, 2.0, 3.0)])
@@ -50,24 +41,6 @@ def test_series_rlc_dc_gain_capacitor_takes_the_source_voltage():
 
 
 # ----------------------------------------------------------------------------- quarter car
-QUARTER_CAR = dict(m_s=400.0, m_u=40.0, k_s=2.0e4, c_s=1.5e3, k_t=2.0e5)
-
-
-def quarter_car(**overrides) -> BondGraph:
-    p = {**QUARTER_CAR, **overrides}
-    return build(
-        "quarter_car",
-        p,
-        [("road", "Sf", {"input": "v_road"}), ("j_tyre", "0", {}), ("tyre", "C", {"stiffness": "k_t"}),
-         ("j_w", "1", {}), ("wheel", "I", {"inertia": "m_u"}), ("j_susp", "0", {}), ("j_rel", "1", {}),
-         ("spring", "C", {"stiffness": "k_s"}), ("damper", "R", {"resistance": "c_s"}), ("j_b", "1", {}),
-         ("body", "I", {"inertia": "m_s"})],
-        [("road", "j_tyre"), ("j_tyre", "tyre"), ("j_tyre", "j_w"), ("j_w", "wheel"), ("j_w", "j_susp"),
-         ("j_susp", "j_rel"), ("j_rel", "spring"), ("j_rel", "damper"), ("j_susp", "j_b"), ("j_b", "body")],
-        {"a_body": ("derivative_of", "body"), "z_body": ("displacement", "j_b")},
-    )
-
-
 def quarter_car_mck(m_s, m_u, k_s, c_s, k_t):
     M = np.diag([m_u, m_s])
     K = np.array([[k_s + k_t, -k_s], [-k_s, k_s]])
@@ -235,17 +208,6 @@ def test_improper_output_force_on_velocity_driven_mass_is_refused():
 
 
 # ---------------------------------------------------------------------------- algebraic loops
-def resistive_loop(R1=2.0, R2=3.0, R3=0.5, L=0.1):
-    return build(
-        "loop",
-        {"R1": R1, "R2": R2, "R3": R3, "L": L},
-        [("V", "Se", {"input": "V"}), ("series", "1", {}), ("r1", "R", {"resistance": "R1"}), ("node", "0", {}),
-         ("r2", "R", {"resistance": "R2"}), ("branch", "1", {}), ("r3", "R", {"resistance": "R3"}),
-         ("l", "I", {"inertia": "L"})],
-        [("V", "series"), ("series", "r1"), ("series", "node"), ("node", "r2"), ("node", "branch"),
-         ("branch", "r3"), ("branch", "l")],
-        {"i": ("flow", ("branch", "l")), "v_node": ("effort", ("node", "r2"))},
-    )
 
 
 @pytest.mark.parametrize(

@@ -16,35 +16,15 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from reference_graphs import build
+from reference_graphs import build, resistive_loop, rlc
 from reference_graphs import pendulum as reference_pendulum
+from reference_graphs import quarter_car as reference_quarter_car
 
 from bondgraph import BondGraph
 
 
-def rlc() -> BondGraph:
-    return build(
-        "rlc",
-        {"R": 2.0, "L": 0.5, "Cap": 1e-2},
-        [("V", "Se", {"input": "V"}), ("loop", "1", {}), ("r", "R", {"resistance": "R"}),
-         ("l", "I", {"inertia": "L"}), ("c", "C", {"compliance": "Cap"})],
-        [("V", "loop"), ("loop", "r"), ("loop", "l"), ("loop", "c")],
-        {"i": ("flow", ("loop", "l")), "v_c": ("effort", ("loop", "c"))},
-    )
-
-
 def quarter_car() -> BondGraph:
-    return build(
-        "quarter_car",
-        dict(m_s=400.0, m_u=40.0, k_s=2.0e4, c_s=1.5e3, k_t=2.0e5),
-        [("road", "Sf", {"input": "v_road"}), ("j_tyre", "0", {}), ("tyre", "C", {"stiffness": "k_t"}),
-         ("j_w", "1", {}), ("wheel", "I", {"inertia": "m_u"}), ("j_susp", "0", {}), ("j_rel", "1", {}),
-         ("spring", "C", {"stiffness": "k_s"}), ("damper", "R", {"resistance": "c_s"}), ("j_b", "1", {}),
-         ("body", "I", {"inertia": "m_s"})],
-        [("road", "j_tyre"), ("j_tyre", "tyre"), ("j_tyre", "j_w"), ("j_w", "wheel"), ("j_w", "j_susp"),
-         ("j_susp", "j_rel"), ("j_rel", "spring"), ("j_rel", "damper"), ("j_susp", "j_b"), ("j_b", "body")],
-        {"a_body": ("derivative_of", "body"), "z_body": ("displacement", "j_b"), "tyre_force": ("effort", ("j_tyre", "tyre"))},
-    )
+    return reference_quarter_car(tyre_force=True)
 
 
 def dc_motor() -> BondGraph:
@@ -93,19 +73,6 @@ def driven_bar() -> BondGraph:
         [("drive", "half_u"), ("half_u", "centre"), ("end", "half_v"), ("half_v", "centre"), ("centre", "bar"),
          ("end", "mass1"), ("end", "spring")],
         {"x1": ("state", "spring"), "v1": ("flow", ("end", "mass1"))},
-    )
-
-
-def resistive_loop() -> BondGraph:
-    return build(
-        "loop",
-        {"R1": 2.0, "R2": 3.0, "R3": 0.5, "L": 0.1},
-        [("V", "Se", {"input": "V"}), ("series", "1", {}), ("r1", "R", {"resistance": "R1"}), ("node", "0", {}),
-         ("r2", "R", {"resistance": "R2"}), ("branch", "1", {}), ("r3", "R", {"resistance": "R3"}),
-         ("l", "I", {"inertia": "L"})],
-        [("V", "series"), ("series", "r1"), ("series", "node"), ("node", "r2"), ("node", "branch"),
-         ("branch", "r3"), ("branch", "l")],
-        {"i": ("flow", ("branch", "l")), "v_node": ("effort", ("node", "r2"))},
     )
 
 

@@ -23,6 +23,58 @@ def build(name: str, parameters: dict, elements: list, bonds: list, outputs: dic
     return g
 
 
+def rlc(R: float = 2.0, L: float = 0.5, C: float = 1e-2) -> BondGraph:
+    """Series RLC driven by a voltage ``V``: R (Ω), L (H), C (F); outputs the current and the
+    capacitor voltage."""
+    return build(
+        "rlc",
+        {"R": R, "L": L, "Cap": C},
+        [("V", "Se", {"input": "V"}), ("loop", "1", {}), ("r", "R", {"resistance": "R"}),
+         ("l", "I", {"inertia": "L"}), ("c", "C", {"compliance": "Cap"})],
+        [("V", "loop"), ("loop", "r"), ("loop", "l"), ("loop", "c")],
+        {"i": ("flow", ("loop", "l")), "v_c": ("effort", ("loop", "c"))},
+    )
+
+
+QUARTER_CAR = dict(m_s=400.0, m_u=40.0, k_s=2.0e4, c_s=1.5e3, k_t=2.0e5)
+"""Quarter car: sprung and unsprung mass (kg), suspension stiffness (N/m) and damping (N s/m),
+tyre stiffness (N/m)."""
+
+
+def quarter_car(tyre_force: bool = False, **overrides: float) -> BondGraph:
+    """Quarter car on a road velocity input ``v_road``; outputs body acceleration and
+    displacement, and (``tyre_force``) the tyre force."""
+    p = {**QUARTER_CAR, **overrides}
+    outputs = {"a_body": ("derivative_of", "body"), "z_body": ("displacement", "j_b")}
+    if tyre_force:
+        outputs["tyre_force"] = ("effort", ("j_tyre", "tyre"))
+    return build(
+        "quarter_car",
+        p,
+        [("road", "Sf", {"input": "v_road"}), ("j_tyre", "0", {}), ("tyre", "C", {"stiffness": "k_t"}),
+         ("j_w", "1", {}), ("wheel", "I", {"inertia": "m_u"}), ("j_susp", "0", {}), ("j_rel", "1", {}),
+         ("spring", "C", {"stiffness": "k_s"}), ("damper", "R", {"resistance": "c_s"}), ("j_b", "1", {}),
+         ("body", "I", {"inertia": "m_s"})],
+        [("road", "j_tyre"), ("j_tyre", "tyre"), ("j_tyre", "j_w"), ("j_w", "wheel"), ("j_w", "j_susp"),
+         ("j_susp", "j_rel"), ("j_rel", "spring"), ("j_rel", "damper"), ("j_susp", "j_b"), ("j_b", "body")],
+        outputs,
+    )
+
+
+def resistive_loop(R1: float = 2.0, R2: float = 3.0, R3: float = 0.5, L: float = 0.1) -> BondGraph:
+    """Voltage source, R1 in series, R2 shunt, then R3 + L: an algebraic loop R1–R2 (Ω, H)."""
+    return build(
+        "loop",
+        {"R1": R1, "R2": R2, "R3": R3, "L": L},
+        [("V", "Se", {"input": "V"}), ("series", "1", {}), ("r1", "R", {"resistance": "R1"}), ("node", "0", {}),
+         ("r2", "R", {"resistance": "R2"}), ("branch", "1", {}), ("r3", "R", {"resistance": "R3"}),
+         ("l", "I", {"inertia": "L"})],
+        [("V", "series"), ("series", "r1"), ("series", "node"), ("node", "r2"), ("node", "branch"),
+         ("branch", "r3"), ("branch", "l")],
+        {"i": ("flow", ("branch", "l")), "v_node": ("effort", ("node", "r2"))},
+    )
+
+
 def pendulum(m: float = 1.3, L: float = 0.8, grav: float = 9.81, c: float = 0.0) -> BondGraph:
     """Point mass m (kg) on a massless rod L (m): joint rate θ̇, inertia m L², gravity through
     MTF(L sin θ), viscous joint friction c (N m s), an input torque ``tau`` (N m)."""
