@@ -79,8 +79,8 @@ class State:
 
 @dataclass(frozen=True, slots=True)
 class _LoopPlan:
-    tears: list  # variables made unknowns of the small system (symbolic evaluation)
-    order: list  # the block's other variables, each after its dependencies in the block
+    tears: list | None  # variables made unknowns of the small system (None: not torn, numeric)
+    order: list | None  # the block's other variables, each after its dependencies in the block
     linear: bool  # no nonlinear term and no derivative of a variable of the block
 
 
@@ -135,9 +135,10 @@ class Formulation:
         # signals appear in coefficients only through a modulated TF/GY and in the "nonlinear" terms
         # of modulated sources (model checks keep them out of every other constitutive value):
         # elsewhere the dependencies are just the referenced variables
-        dynamic = set(self._signal_symbol) | set(self._input_symbol)
+        self._dynamic = set(self._signal_symbol) | set(self._input_symbol)  # signal and input symbols
+        self._signal_cache: dict[sympy.Expr, tuple[sympy.Symbol, ...]] = {}
         self._modulated_coefficients = any(
-            e.kind in ("MTF", "MGY") and e.value.free_symbols & dynamic for e in graph.elements.values()
+            e.kind in ("MTF", "MGY") and e.value.free_symbols & self._dynamic for e in graph.elements.values()
         )
         self.linear = self._is_linear()
         self._deps = {}
@@ -395,11 +396,9 @@ class Formulation:
     # ------------------------------------------------------------------ structure checks
     def _signals_in(self, expr: sympy.Expr) -> tuple[sympy.Symbol, ...]:
         """Signal and input symbols of a coefficient (cached: a graph has few distinct ones)."""
-        cache = self.__dict__.setdefault("_signal_cache", {})
-        found = cache.get(expr)
+        found = self._signal_cache.get(expr)
         if found is None:
-            dynamic = self.__dict__.setdefault("_dynamic", set(self._signal_symbol) | set(self._input_symbol))
-            found = cache[expr] = tuple(sorted((s for s in expr.free_symbols if s in dynamic), key=str))
+            found = self._signal_cache[expr] = tuple(sorted((s for s in expr.free_symbols if s in self._dynamic), key=str))
         return found
 
     def _dependencies(self, var: Var) -> list[Var]:
@@ -423,7 +422,7 @@ class Formulation:
 
     def nonlinear_elements(self) -> list[str]:
         """Elements whose modulus or value is not linear in the signals (empty for linear graphs)."""
-        dynamic = set(self._signal_symbol) | set(self._input_symbol)
+        dynamic = self._dynamic
         names = []
         for name, e in self.graph.elements.items():
             if e.kind in ("MTF", "MGY") and isinstance(e.value, sympy.Expr) and e.value.free_symbols & dynamic:
@@ -451,27 +450,29 @@ class Formulation:
                     values[block[0]] = algebra.combine(terms, values, self)
             else:
                 plan = plans.get(i)
-                if plan is None:
-                    plan = plans[i] = self._loop_plan(block)
+                if plan is None or algebra.tearing and plan.tears is None:
+                    plan = plans[i] = self._loop_plan(block, algebra.tearing)
                 values.update(algebra.solve_loop(block, plan, equations, values, evaluate, self))
         rates = [evaluate(terms) for terms in self._rates]
         return values, rates
 
-    def _loop_plan(self, block: list[Var]) -> _LoopPlan:
-        """Tearing and linearity of a loop block (see :func:`_tearing`), worked out once.
+    def _loop_plan(self, block: list[Var], torn: bool) -> _LoopPlan:
+        """Linearity of a loop block and, if ``torn``, its tearing (see :func:`_tearing`).
 
         The tearing is found on the block's shape (who uses whom, by position in the block) and
         kept: the many identical loops of a repeated sub-model are torn once.
         """
         position = {var: k for k, var in enumerate(block)}
-        shape = tuple(tuple(sorted({position[d] for d in self._deps[var] if d in position})) for var in block)
-        torn = self._tearing_by_shape.get(shape)
-        if torn is None:
-            torn = self._tearing_by_shape[shape] = _tearing(list(range(len(block))), dict(enumerate(shape)))
         linear = not any(
             t.kind == "nonlinear" or t.kind == "dvar" and t.ref in position for var in block for t in self._equations[var]
         )
-        tears, order = torn
+        if not torn:
+            return _LoopPlan(None, None, linear)
+        shape = tuple(tuple(sorted({position[d] for d in self._deps[var] if d in position})) for var in block)
+        tearing = self._tearing_by_shape.get(shape)
+        if tearing is None:
+            tearing = self._tearing_by_shape[shape] = _tearing(list(range(len(block))), dict(enumerate(shape)))
+        tears, order = tearing
         return _LoopPlan([block[k] for k in tears], [block[k] for k in order], linear)
 
     def loop_elements(self, block: list[Var]) -> list[str]:
@@ -879,6 +880,8 @@ def _condition_number(matrix: np.ndarray) -> float:
 class _Algebra:
     """How values are represented during the walk (see the subclasses)."""
 
+    tearing = False  # whether its loops need a tearing plan (see :meth:`_LinearAlgebra.solve_loop`)
+
     def combine(self, terms: list[_Term], values: dict[Var, Any], formulation: Formulation):
         """The value of a defining equation: the sum of its terms."""
         total = self.zero()
@@ -959,8 +962,6 @@ class _LinearAlgebra(_Algebra):
                 )
             out[("d" + kind, i)] = v
         return out
-
-    tearing = False  # solve loops by tearing (symbolic) or as one pivoted block (numeric)
 
     def solve_loop(self, block, plan, equations, values, evaluate, formulation):
         """Solve one algebraic-loop block ``v = C v + r`` (see :meth:`_solve_whole`, :meth:`_solve_torn`)."""
@@ -1152,6 +1153,7 @@ class _NumericAlgebra(_LinearAlgebra):
 class _SymbolicAlgebra(_LinearAlgebra):
     def __init__(self, sample: dict[sympy.Symbol, float] | None = None) -> None:
         self.sample = sample or {}
+        self.cancelled: dict[sympy.Expr, sympy.Expr] = {}  # repeated loops repeat their coefficients
 
     def _identically_zero(self, expr: sympy.Expr) -> bool:
         """Zero for all parameter values? A nonzero value at the defaults settles it cheaply."""
@@ -1187,12 +1189,11 @@ class _SymbolicAlgebra(_LinearAlgebra):
     def finish(self, value: dict) -> dict:
         """Each coefficient as one cancelled fraction (``R2/(R1 + R2)``, not ``1 - R1/(R2 (R1/R2 + 1))``):
         simpler code, and no division by a parameter that may be zero."""
-        cancelled = self.__dict__.setdefault("_cancelled", {})  # repeated loops repeat their coefficients
         out = {}
         for key, v in value.items():
-            c = cancelled.get(v)
+            c = self.cancelled.get(v)
             if c is None:
-                c = cancelled[v] = sympy.cancel(v)
+                c = self.cancelled[v] = sympy.cancel(v)
             if c != 0:
                 out[key] = c
         return out
